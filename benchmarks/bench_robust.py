@@ -9,12 +9,14 @@
 3. ``--grid N``: the shipped ``robust-crowning`` study against a brute-force grid of N points
    per free parameter on the same robust objective and constraints (the study machinery with
    the ``grid`` sampler, no pruning, ``--processes`` workers), and the shipped optimiser
-   (TPE, its pruning and warm start) with at most 10 % of the grid's evaluations: is its
-   best within 2 % of the grid's?
+   (its convex and static warm starts, TPE, its pruning) with at most 10 % of the grid's
+   trials: is its best within 2 % of the grid's, and what does it cost against the grid
+   (trial durations, plus the static step's mesh-only search)? ``--keep DIR`` keeps the
+   grid's storage, so a second run resumes it instead of evaluating it again.
 
     .venv/bin/python benchmarks/bench_robust.py
     .venv/bin/python benchmarks/bench_robust.py --designs 2 --trials 12
-    .venv/bin/python benchmarks/bench_robust.py --no-ratio --grid 4 --seeds 1 2
+    .venv/bin/python benchmarks/bench_robust.py --no-ratio --grid 4 --seeds 1 2 3 --keep runs/bench-grid
 
 Every timed evaluation is of a design not evaluated before (repeat r shifts the TPM amount
 by r nm), so no content-keyed cache of an earlier evaluation answers it: each is what a new
@@ -61,36 +63,54 @@ def study_file(folder: Path, samples: int, loads: bool = True) -> Path:
     return path
 
 
+def _evaluation_seconds(study) -> float:
+    """Sum of the trials' durations [s]: what the evaluations cost (a resumed grid too)."""
+    return sum(t.duration.total_seconds() for t in study.trials if t.duration is not None)
+
+
 def grid_comparison(points: int, processes: int, seeds, work: Path) -> None:
     """Section 3 of the module docstring: print the grid's best and each optimiser run's."""
     from dataclasses import replace
 
     from bevelmod.optimise import load_study_file, run_study
     from bevelmod.optimise.outputs import best_trials
+    from bevelmod.optimise.robust import scenario_set
+    from bevelmod.optimise.static_start import static_start_params
     spec = load_study_file(ROOT / "studies" / "robust-crowning.toml")
     objective = spec.objectives[0].name
     count = points ** len(spec.free)
     grid = replace(spec, output=work / "grid", search=replace(spec.search, sampler="grid", grid_points=points,
-                                                               trials=count, pruning="none", warm_start="none"))
-    start = time.perf_counter()
-    study = run_study(grid, workers=processes, quiet=True, outputs=False)
-    seconds = time.perf_counter() - start
+                                                               trials=count, pruning="none", warm_start=()))
+    study = run_study(grid, workers=processes, quiet=True, outputs=False)  # a kept grid resumes: nothing new
+    grid_cost = _evaluation_seconds(study)
     best = best_trials(study, grid)[0]
     print(f"\n# robust-crowning against a grid of {points} points per free parameter ({count} designs, "
-          f"{processes} workers): best {objective} {best.value:.4f} um at {best.params}; {seconds:.0f} s")
+          f"{processes} workers): best {objective} {best.value:.4f} um at {best.params}; its evaluations "
+          f"{grid_cost:.0f} s (sum of the trials' durations)")
     budget = count // 10
-    print("\n| seed | optimiser best [um] | grid best [um] | ratio | trials (complete+pruned) | % of grid | "
-          "within 2 % | crown [um] |")
-    print("|---|---|---|---|---|---|---|---|")
+    print(f"\nThe shipped optimiser ({'+'.join(spec.search.warm_start)} warm starts, {spec.search.sampler}, "
+          f"{spec.search.pruning} pruning) with {budget} trials, the warm starts among them; cost = its trials' "
+          "durations plus the static step's mesh-only search (timed on its own), against the grid's.\n")
+    print("| seed | optimiser best [um] | grid best [um] | ratio | within 2 % | trials (complete+pruned) | "
+          "% of grid's trials | static step's design [um] | static search [s] | cost [s] (% of grid's) | crown [um] |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for seed in seeds:
         run = replace(spec, output=work / f"tpe-{seed}", search=replace(spec.search, seed=seed, trials=budget))
+        shutil.rmtree(run.output, ignore_errors=True)  # each run anew
         found = run_study(run, quiet=True, outputs=False)
+        start = time.perf_counter()
+        static_start_params(run, scenario_set(found, run))
+        search = time.perf_counter() - start
         mine = best_trials(found, run)[0]
         states = [t.state for t in found.trials]
         complete = states.count(optuna.trial.TrialState.COMPLETE)
         pruned = states.count(optuna.trial.TrialState.PRUNED)
-        print(f"| {seed} | {mine.value:.4f} | {best.value:.4f} | {mine.value / best.value:.3f} | {complete}+{pruned} "
-              f"| {100.0 * len(states) / count:.1f} | {'yes' if mine.value <= 1.02 * best.value else 'no'} "
+        static = next((t for t in found.trials if t.user_attrs.get("warm_start") == "static"), None)
+        cost = _evaluation_seconds(found) + search
+        print(f"| {seed} | {mine.value:.4f} | {best.value:.4f} | {mine.value / best.value:.3f} "
+              f"| {'yes' if mine.value <= 1.02 * best.value else 'no'} | {complete}+{pruned} "
+              f"| {100.0 * len(states) / count:.1f} | {'-' if static is None else f'{static.value:.4f}'} "
+              f"| {search:.0f} | {cost:.0f} ({100.0 * cost / grid_cost:.1f} %) "
               f"| {mine.params.get('lcr.amount_um', 0.0):.2f} |", flush=True)
 
 
@@ -114,6 +134,8 @@ def main(argv=None) -> int:
     parser.add_argument("--grid", type=int, default=0, help="section 3: grid points per free parameter (0: skip)")
     parser.add_argument("--processes", type=int, default=2, help="workers of the grid (default 2)")
     parser.add_argument("--seeds", type=int, nargs="*", default=[1, 2], help="optimiser seeds of section 3")
+    parser.add_argument("--keep", type=Path, default=None,
+                        help="work in this folder and keep it: a grid run there before resumes (not evaluated again)")
     args = parser.parse_args(argv)
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     import warnings
@@ -122,14 +144,15 @@ def main(argv=None) -> int:
     from bevelmod.optimise.robust import RobustEvaluator
     from bevelmod.optimise.scenarios import draw_scenarios
 
-    work = Path(tempfile.mkdtemp(prefix="bench-robust-"))
+    work = args.keep or Path(tempfile.mkdtemp(prefix="bench-robust-"))
+    work.mkdir(parents=True, exist_ok=True)
     try:
         if args.grid:
             grid_comparison(args.grid, args.processes, args.seeds, work)
         if args.no_ratio:
             return 0
-        (work / "16").mkdir()
-        (work / "1").mkdir()
+        (work / "16").mkdir(exist_ok=True)
+        (work / "1").mkdir(exist_ok=True)
         robust = load_study_file(study_file(work / "16", samples=4))
         single = load_study_file(study_file(work / "1", samples=1, loads=False))
         evaluators = {n: RobustEvaluator(s, draw_scenarios(s.scenarios)) for n, s in ((16, robust), (1, single))}
@@ -160,6 +183,7 @@ def main(argv=None) -> int:
         print("|---|---|---|---|---|---|---|---|---|---|")
         for label, folder, samples, loads in (("nominal (1 scenario)", work / "n", 1, False),
                                               ("robust (16 scenarios)", work / "r", 4, True)):
+            shutil.rmtree(folder, ignore_errors=True)
             folder.mkdir()
             spec = load_study_file(study_file(folder, samples=samples, loads=loads))
             from dataclasses import replace
@@ -177,7 +201,8 @@ def main(argv=None) -> int:
             print(f"| {label} | {len(states)} | {complete} | {pruned} | {mean_swept} | {replayed} | {wall:.0f} "
                   f"| {cpu:.0f} | {len(states) / wall * 60:.1f} | {len(states) / cpu * 60:.1f} |", flush=True)
     finally:
-        shutil.rmtree(work, ignore_errors=True)
+        if args.keep is None:
+            shutil.rmtree(work, ignore_errors=True)
     return 0
 
 

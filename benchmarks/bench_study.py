@@ -102,7 +102,7 @@ def main(argv=None) -> int:
         rows = []
         for seed in args.seeds:
             for warm in ("none", "convex"):
-                s = replace(spec, search=replace(spec.search, seed=seed, warm_start=warm))
+                s = replace(spec, search=replace(spec.search, seed=seed, warm_start=() if warm == "none" else (warm,)))
                 study, seconds = run(s, work / f"opt-{seed}-{warm}")
                 complete, pruned = _evaluations(study)
                 rows.append((seed, warm, study.best_value, complete, pruned, seconds))

@@ -116,8 +116,9 @@ def _print_best(best: dict, trials: int) -> None:
     """A table: one column per design (baseline, warm start, the ``[[compare]]`` designs, the
     best ...), one row per parameter and metric (a robust study's aggregates and spread
     included), then whether each design is feasible."""
+    from ..optimise.outputs import warm_start_designs, warm_start_label
     designs = [best["baseline"]] if best["baseline"] else []
-    designs += [best["warm_start"]] if best.get("warm_start") else []
+    designs += [{**d, "label": warm_start_label(d)} for d in warm_start_designs(best)]
     designs += best.get("compare") or []
     chosen = best.get("best")
     designs += chosen if isinstance(chosen, list) else ([chosen] if chosen else [])
@@ -146,8 +147,7 @@ def _print_best(best: dict, trials: int) -> None:
     for d in designs:
         rows.extend(k for k in d["metrics"] if k not in rows)
     best_ones = [] if best.get("kind") == "cases" else (chosen if isinstance(chosen, list) else [chosen])
-    labels = [d["label"] + (f" (trial {d['trial']})" if d["label"] == "warm-start" else "")
-              for d in designs]
+    labels = [d["label"] for d in designs]
     labels = [("best " if any(d is b for b in best_ones) else "") + lab for d, lab in zip(designs, labels)]
     sizes = [max(14, len(lab)) for lab in labels]
     width = max([len(r) for r in rows] + [10])

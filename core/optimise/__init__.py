@@ -9,7 +9,8 @@ The surface is small and hands you optuna's own objects::
 
 :func:`evaluate` is one design through the pipeline; :func:`create_study` opens (or
 resumes) the optuna study of a spec without running it; :func:`flatten_ste` and
-:func:`warm_start_params` are the convex design step (:mod:`bevelmod.optimise.convex`).
+:func:`warm_start_params` are the convex design step (:mod:`bevelmod.optimise.convex`),
+:func:`static_start_params` the static design step (:mod:`bevelmod.optimise.static_start`).
 """
 
 from .convex import flatten_ste, warm_start_params
@@ -18,6 +19,7 @@ from .outputs import trials_frame, write_outputs
 from .pipeline import evaluate
 from .run import create_study, run_study
 from .spec import StudySpec, load_study_file
+from .static_start import static_start_params
 
 __all__ = [
     "Objective",
@@ -29,6 +31,7 @@ __all__ = [
     "objective_registry",
     "reset_objectives",
     "run_study",
+    "static_start_params",
     "trials_frame",
     "warm_start_params",
     "write_outputs",

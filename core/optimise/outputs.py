@@ -12,8 +12,9 @@
     ``warm_start``.
 ``best.json``
     ``{"study", "objectives", "best": DESIGN (or a list: the Pareto set), "baseline": DESIGN,
-    "warm_start": DESIGN or null, "compare": [DESIGN, ...]}`` (the convex warm start's trial;
-    the ``[[compare]]`` designs, each with its ``note``); a DESIGN holds ``label``, ``trial``, ``params``, ``modifications``, ``metrics``,
+    "warm_start": DESIGN or null, "warm_starts": [DESIGN, ...], "compare": [DESIGN, ...]}`` (the
+    first warm-start trial; every warm-start trial with its ``step``; the ``[[compare]]``
+    designs, each with its ``note``); a DESIGN holds ``label``, ``trial``, ``params``, ``modifications``, ``metrics``,
     ``feasible`` and the names of its ``sweep``/``modes``/``mesh`` tables.
 ``sweeps/<label>.csv``, ``modes/<label>.csv``, ``mesh/<label>.csv``, ``peaks/<label>.csv``, ``campbell/<label>.csv``
     the baseline's and each best design's DTE sweep (``SweepResult.to_frame()``), modes
@@ -218,7 +219,7 @@ def write_outputs(study: optuna.Study, spec: StudySpec, folder: str | Path, *, s
     if "error" in baseline_attr:  # it did not converge: no value (docs/columns.md, best.json error)
         baseline["error"] = baseline_attr["error"]
     best = [_trial_record(t, spec) for t in best_trials(study, spec)]
-    warm = warm_start_trial(study)
+    warm = warm_start_trials(study)
     compare = [{**design_record(e["label"], None, e["params"], spec.modifications_for(e["params"]), e["metrics"],
                                 e["feasible"]), "note": e.get("note", ""), **({"error": e["error"]} if "error" in e else {})}
                for e in study.user_attrs.get("compare") or ()]
@@ -238,7 +239,8 @@ def write_outputs(study: optuna.Study, spec: StudySpec, folder: str | Path, *, s
         "trials": {k.lower(): v for k, v in counts.items() if v},
         "best": best if spec.multi_objective else (best[0] if best else None),
         "baseline": baseline,
-        "warm_start": None if warm is None else _trial_record(warm, spec, "warm-start"),
+        "warm_start": _trial_record(warm[0], spec, "warm-start") if warm else None,
+        "warm_starts": [{**_trial_record(t, spec, "warm-start"), "step": t.user_attrs["warm_start"]} for t in warm],
         "compare": compare,
     }
     if spec.scenarios is not None:
@@ -263,9 +265,24 @@ def _trial_record(t, spec: StudySpec, label: str | None = None) -> dict:
                          _trial_metrics(t, spec), complete and t.user_attrs.get("feasible", True))
 
 
-def warm_start_trial(study: optuna.Study):
-    """The trial the convex warm start enqueued (``warm_start`` user attribute), or None."""
-    return next((t for t in study.get_trials(deepcopy=False) if t.user_attrs.get("warm_start")), None)
+def warm_start_trials(study: optuna.Study) -> list:
+    """The trials the design steps of ``[search] warm_start`` enqueued (``warm_start`` user
+    attribute: the step), in trial order."""
+    return [t for t in study.get_trials(deepcopy=False) if t.user_attrs.get("warm_start")]
+
+
+def warm_start_designs(best: dict) -> list[dict]:
+    """best.json's warm-start DESIGNs, each with its ``step`` (``warm_starts``; a best.json
+    written before it: its ``warm_start``)."""
+    if best.get("warm_starts") is not None:
+        return list(best["warm_starts"])
+    return [{**best["warm_start"], "step": "convex"}] if best.get("warm_start") else []
+
+
+def warm_start_label(design: dict, spaced: bool = False) -> str:
+    """``warm-start <step> (trial N)`` (``spaced``: ``warm start ...``, the dashboard's words)."""
+    word = "warm start" if spaced else "warm-start"
+    return f"{word} {design.get('step', 'convex')} (trial {design['trial']})"
 
 
 def _write_design_tables(spec: StudySpec, folder: Path, record: dict, modifications) -> None:
@@ -332,10 +349,13 @@ def check_best_shape(document, source: str) -> None:
             raise InputError(f"best.json trials.{state}", count, "must be an integer count", source)
     designs = document["best"] if isinstance(document["best"], list) else [document["best"]]
     compare = document.get("compare", [])
-    if not isinstance(compare, list) or not isinstance(document.get("warm_start"), dict | type(None)):
-        raise InputError("best.json compare", compare, "must be a JSON array of designs (and warm_start an "
-                         "object or null)", source)
+    warm = document.get("warm_starts", [])
+    if not isinstance(compare, list) or not isinstance(warm, list) \
+            or not isinstance(document.get("warm_start"), dict | type(None)):
+        raise InputError("best.json compare", compare, "must be a JSON array of designs (and warm_starts an "
+                         "array, warm_start an object or null)", source)
     named = [("best.json baseline", document["baseline"]), ("best.json warm_start", document.get("warm_start"))] \
+        + [(f"best.json warm_starts[{i}]", d) for i, d in enumerate(warm)] \
         + [(f"best.json best[{i}]", d) for i, d in enumerate(designs)] \
         + [(f"best.json compare[{i}]", d) for i, d in enumerate(compare)]
     for field, design in named:

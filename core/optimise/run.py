@@ -298,20 +298,31 @@ def _ensure_baseline(study: optuna.Study, spec: StudySpec) -> dict:
 
 
 def _warm_start(study: optuna.Study, spec: StudySpec, folder: Path) -> None:
-    """Enqueue the convex design step's parameters as the first trial (new studies only).
+    """Enqueue the results of the design steps of ``[search] warm_start`` as the first trials,
+    in order (new studies only): the convex step (:mod:`.convex`), the static step
+    (:mod:`.static_start`, over the study's scenario set).
 
     Once per study: the check and the enqueue hold a lock in the output folder, so two
-    processes started at once on the same new study do not both enqueue it.
+    processes started at once on the same new study do not both enqueue them.
     """
-    if spec.search.warm_start != "convex":
+    if not spec.search.warm_start:
         return
     with file_lock(folder / ".warm-start.lock"):
         if study.get_trials(deepcopy=False):
             return
-        from .convex import warm_start_params
-        params = warm_start_params(spec)
-        if params:
-            study.enqueue_trial(params, user_attrs={"warm_start": "convex"})
+        for step in spec.search.warm_start:
+            if step == "convex":
+                from .convex import warm_start_params
+                params = warm_start_params(spec)
+            else:
+                from .static_start import static_start_params
+                scenarios = None
+                if spec.scenarios is not None:
+                    from .robust import scenario_set
+                    scenarios = scenario_set(study, spec)
+                params = static_start_params(spec, scenarios)
+            if params:
+                study.enqueue_trial(params, user_attrs={"warm_start": step})
 
 
 def _grid_exhausted(study: optuna.Study) -> bool:

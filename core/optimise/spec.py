@@ -45,12 +45,14 @@ SAMPLERS = ("tpe", "cmaes", "gp", "nsga2", "random", "grid")
 #: multi-fidelity pruning rules of ``[search].pruning``
 PRUNING = ("bound", "percentile", "none")
 DIRECTIONS = ("minimize", "maximize")
-WARM_STARTS = ("none", "convex")
+WARM_STARTS = ("none", "convex", "static")
 #: sampler seeds accepted (file key search.seed and --seed): numpy's 32-bit range
 SEED_RANGE = (0, 2**32 - 1)
 #: search.grid_points at most; the grid sampler's whole grid at most MAX_GRID designs
 MAX_GRID_POINTS = 1000
 MAX_GRID = 100_000
+#: search.static_trials at most (each a mesh-only evaluation of every scenario)
+MAX_STATIC_TRIALS = 1000
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
 
 
@@ -153,7 +155,9 @@ class SearchOptions:
     grid_points: int = 5  #: grid sampler: points per free parameter [-]
     pruning: str = "bound"  #: one of :data:`PRUNING`
     prune_percentile: float = 50.0  #: ``percentile`` pruning keeps trials in this best percentile [%]
-    warm_start: str = "none"  #: ``convex``: enqueue the convex design step's result first
+    #: design steps whose results are enqueued first, in order (``convex``, ``static``; empty: none)
+    warm_start: tuple[str, ...] = ()
+    static_trials: int = 48  #: evaluations of the ``static`` step's mesh-only search [-]
     population: int = 16  #: NSGA-II population size [-]
 
 
@@ -369,11 +373,24 @@ def _search(t: Table, seed_default: int = 0) -> SearchOptions:
         pruning=t.string("pruning", d.pruning, choices=PRUNING),
         prune_percentile=t.number("prune_percentile", d.prune_percentile, low=0.0, high=100.0,
                                   low_open=True),
-        warm_start=t.string("warm_start", d.warm_start, choices=WARM_STARTS),
+        warm_start=_warm_starts(t),
+        static_trials=t.integer("static_trials", d.static_trials, low=4, high=MAX_STATIC_TRIALS),
         population=t.integer("population", d.population, low=2),
     )
     t.finish()
     return s
+
+
+def _warm_starts(t: Table) -> tuple[str, ...]:
+    """``warm_start``: one step or an array of distinct steps (:data:`WARM_STARTS`), run in order."""
+    value = t.array("warm_start", []) if isinstance(t.data.get("warm_start"), list) else \
+        [t.string("warm_start", "none", choices=WARM_STARTS)]
+    allowed = "must be one of " + ", ".join(map(repr, WARM_STARTS)) + ", or an array of distinct steps " \
+        "from 'convex', 'static'"
+    if not value or len(set(map(str, value))) != len(value) or (len(value) > 1 and "none" in value) or \
+            any(not isinstance(v, str) or v not in WARM_STARTS for v in value):
+        raise t.error("warm_start", value, allowed)
+    return tuple(v for v in value if v != "none")
 
 
 def _objectives(table: Table) -> tuple[ObjectiveChoice, ...]:
@@ -482,8 +499,9 @@ def study_from_table(table: Table, source: Path) -> StudySpec:
     if search.sampler == "gp" and importlib.util.find_spec("torch") is None:
         raise InputError("search.sampler", "gp", "optuna's GPSampler needs PyTorch (pip install 'bevelmod[gp]'); "
                          "use tpe or cmaes otherwise", str(source))
-    if search.warm_start == "convex" and len(objectives) > 1:
-        raise InputError("search.warm_start", "convex", "applies to single-objective studies", str(source))
+    if search.warm_start and len(objectives) > 1:
+        raise InputError("search.warm_start", list(search.warm_start), "applies to single-objective studies",
+                         str(source))
     if search.sampler == "grid":
         check_grid(free, search, str(source))
     if "resonance_margin_pct" in [o.name for o in objectives] + [b.metric for b in constraints] \

@@ -186,9 +186,10 @@ def read_study_folder(folder: str | Path, *, mesh: bool = True) -> tuple[list[De
 
 
 def _references(best: dict) -> tuple[DesignResult, ...]:
-    """The warm start and the ``[[compare]]`` designs of best.json, for the summary table."""
-    warm = best.get("warm_start")
-    designs = ([{**warm, "label": f"warm start (trial {warm['trial']})"}] if warm else []) + list(best.get("compare") or [])
+    """The warm starts and the ``[[compare]]`` designs of best.json, for the summary table."""
+    from ..optimise.outputs import warm_start_designs, warm_start_label
+    designs = [{**d, "label": warm_start_label(d, spaced=True)} for d in warm_start_designs(best)] \
+        + list(best.get("compare") or [])
     return tuple(DesignResult(label=str(d["label"]), params=d.get("params") or {},
                               metrics={k: v for k, v in (d.get("metrics") or {}).items() if isinstance(v, int | float)})
                  for d in designs)
@@ -202,6 +203,7 @@ def _best_designs(best: dict) -> list[dict]:
 def _robust_parts(folder: Path, spec, best: dict, info: dict, notes: list[str]) -> RobustParts | None:
     """The spread over the scenarios (scenarios.csv) of the baseline, the warm start, the
     compare designs and the best designs, and the best design at its worst scenario."""
+    from ..optimise.outputs import warm_start_designs, warm_start_label
     frame = _read_table(folder / "scenarios.parquet")
     frame = _read_table(folder / "scenarios.csv") if frame is None else frame
     if frame is None or "design" not in frame:
@@ -210,8 +212,7 @@ def _robust_parts(folder: Path, spec, best: dict, info: dict, notes: list[str]) 
     if "counted" in frame:
         frame = frame[frame["counted"].astype(bool)]
     rows = {"baseline": "baseline"}
-    if best.get("warm_start"):
-        rows[f"warm start (trial {best['warm_start']['trial']})"] = f"trial-{best['warm_start']['trial']}"
+    rows.update({warm_start_label(d, spaced=True): f"trial-{d['trial']}" for d in warm_start_designs(best)})
     rows.update({str(d["label"]): str(d["label"]) for d in best.get("compare") or ()})
     chosen = _best_designs(best)
     rows.update({f"best (trial {d['trial']})": f"trial-{d['trial']}" for d in chosen[:MAX_FIGURE_DESIGNS]})

@@ -61,7 +61,7 @@ def test_convex_warm_start_is_enqueued_once_when_two_processes_start_together(tm
     monkeypatch.setattr(convex, "warm_start_params", slow_params)
     spec = load_study_file(study_bowl.write_study(tmp_path, trials=2, extra='\n'))
     from dataclasses import replace
-    spec = replace(spec, search=replace(spec.search, warm_start="convex"))
+    spec = replace(spec, search=replace(spec.search, warm_start=("convex",)))
     folder = tmp_path / "out"
     folder.mkdir()
     url = spec.storage_url(folder)
