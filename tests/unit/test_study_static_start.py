@@ -1,7 +1,8 @@
 """The static design step (``[search] warm_start = "static"``): the lowest loaded STE under
 the study's mesh constraints over its scenarios, enqueued as a trial.
 
-Checked: only the constraints the loaded contact decides take part; the design it returns
+Checked: only the constraints that need no sweep take part (the loaded contact's and the
+modes'); the design it returns
 satisfies them in every scenario where the uncrowned designs (the unmodified pair and the
 convex step's relief) do not; the same seed gives the same design; an impossible constraint
 enqueues nothing; ``warm_start = ["convex", "static"]`` enqueues both, in order, and
@@ -20,7 +21,7 @@ import pytest
 from bevelmod.optimise import load_study_file, run_study, warm_start_params
 from bevelmod.optimise.robust import RobustEvaluator
 from bevelmod.optimise.scenarios import draw_scenarios
-from bevelmod.optimise.static_start import mesh_constraints, proxy_spec, static_start_params
+from bevelmod.optimise.static_start import static_constraints, proxy_spec, static_start_params
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from _scenario_text import load_cases  # noqa: E402
@@ -63,6 +64,7 @@ name = "dte_peak_um"
 pattern_centre_xi = {{ min = -0.5, max = 0.5 }}
 edge_load_fraction = {{ max = {edge} }}
 resonance_margin_pct = {{ min = 1 }}
+dynamic_factor_max = {{ max = 10 }}
 """
 #: its scenarios
 SCENARIOS = load_cases((5, 0.4), (20, 0.6)) + """\
@@ -96,12 +98,14 @@ def spec(tmp_path_factory):
     return study(tmp_path_factory.mktemp("static"))
 
 
-def test_only_the_mesh_constraints_take_part(spec):
-    assert [b.metric for b in spec.constraints] == ["pattern_centre_xi", "edge_load_fraction", "resonance_margin_pct"]
-    assert [b.metric for b in mesh_constraints(spec)] == ["pattern_centre_xi", "edge_load_fraction"]
+def test_only_the_constraints_without_a_sweep_take_part(spec):
+    assert [b.metric for b in spec.constraints] == ["pattern_centre_xi", "edge_load_fraction", "resonance_margin_pct",
+                                                    "dynamic_factor_max"]
+    assert [b.metric for b in static_constraints(spec)] == ["pattern_centre_xi", "edge_load_fraction",
+                                                            "resonance_margin_pct"]
     proxy = proxy_spec(spec)
     assert [(o.name, o.aggregate) for o in proxy.objectives] == [("ste_pp_um", "mean")]
-    assert proxy.needs() == "mesh" and proxy.free == spec.free
+    assert proxy.needs() == "modal" and proxy.free == spec.free
 
 
 def test_the_static_design_is_feasible_where_the_uncrowned_ones_are_not(spec):
