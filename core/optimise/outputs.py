@@ -66,6 +66,8 @@ def study_summary(spec: StudySpec, url: str) -> dict:
         "sampler": spec.search.sampler,
         "seed": spec.search.seed,
         "trials": spec.search.trials,
+        "warm_start": list(spec.search.warm_start),
+        "static_trials": spec.search.static_trials,
         "objectives": [{"name": o.name, "direction": o.direction, "unit": registry.get(o.name).unit,
                         "aggregate": o.aggregate} for o in spec.objectives],
         "params": [{"name": p.name, "law": spec.modifications[p.modification].law,
@@ -279,10 +281,9 @@ def warm_start_designs(best: dict) -> list[dict]:
     return [{**best["warm_start"], "step": "convex"}] if best.get("warm_start") else []
 
 
-def warm_start_label(design: dict, spaced: bool = False) -> str:
-    """``warm-start <step> (trial N)`` (``spaced``: ``warm start ...``, the dashboard's words)."""
-    word = "warm start" if spaced else "warm-start"
-    return f"{word} {design.get('step', 'convex')} (trial {design['trial']})"
+def warm_start_label(design: dict) -> str:
+    """``warm-start <step> (trial N)``: a warm start's name in ``study show`` and the dashboard."""
+    return f"warm-start {design.get('step', 'convex')} (trial {design['trial']})"
 
 
 def _write_design_tables(spec: StudySpec, folder: Path, record: dict, modifications) -> None:

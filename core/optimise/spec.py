@@ -382,15 +382,26 @@ def _search(t: Table, seed_default: int = 0) -> SearchOptions:
 
 
 def _warm_starts(t: Table) -> tuple[str, ...]:
-    """``warm_start``: one step or an array of distinct steps (:data:`WARM_STARTS`), run in order."""
-    value = t.array("warm_start", []) if isinstance(t.data.get("warm_start"), list) else \
-        [t.string("warm_start", "none", choices=WARM_STARTS)]
-    allowed = "must be one of " + ", ".join(map(repr, WARM_STARTS)) + ", or an array of distinct steps " \
-        "from 'convex', 'static'"
-    if not value or len(set(map(str, value))) != len(value) or (len(value) > 1 and "none" in value) or \
-            any(not isinstance(v, str) or v not in WARM_STARTS for v in value):
+    """``warm_start``: ``"none"``, one step, or an array of distinct steps (:data:`WARM_STARTS`
+    but ``none``), run in order."""
+    steps = tuple(w for w in WARM_STARTS if w != "none")
+    allowed = ("must be " + ", ".join(map(repr, WARM_STARTS)) + " or an array of distinct steps from "
+               + ", ".join(map(repr, steps)))
+    value = t.data.get("warm_start", "none")
+    if isinstance(value, list):
+        t.array("warm_start", [])
+    elif isinstance(value, str):
+        t.string("warm_start", "none")
+    else:
         raise t.error("warm_start", value, allowed)
-    return tuple(v for v in value if v != "none")
+    items = value if isinstance(value, list) else [value]
+    for item in items:
+        if not isinstance(item, str) or item not in (WARM_STARTS if isinstance(value, str) else steps):
+            hint = did_you_mean(item, steps) if isinstance(item, str) else ""
+            raise t.error("warm_start", value, allowed + hint)
+    if isinstance(value, list) and (not value or len(set(value)) != len(value)):
+        raise t.error("warm_start", value, allowed)
+    return tuple(v for v in items if v != "none")
 
 
 def _objectives(table: Table) -> tuple[ObjectiveChoice, ...]:
@@ -500,7 +511,8 @@ def study_from_table(table: Table, source: Path) -> StudySpec:
         raise InputError("search.sampler", "gp", "optuna's GPSampler needs PyTorch (pip install 'bevelmod[gp]'); "
                          "use tpe or cmaes otherwise", str(source))
     if search.warm_start and len(objectives) > 1:
-        raise InputError("search.warm_start", list(search.warm_start), "applies to single-objective studies",
+        raise InputError("search.warm_start", table.data.get("search", {}).get("warm_start"),
+                         "applies to single-objective studies; remove it (or set \"none\") for several objectives",
                          str(source))
     if search.sampler == "grid":
         check_grid(free, search, str(source))
@@ -597,9 +609,9 @@ def _compares(table: Table, free: tuple[FreeParameter, ...], modifications) -> t
                 or label != label.strip():
             raise t.error("label", label, f"must be 1 to {MAX_LABEL} printable characters without '/' or "
                                           "leading/trailing blanks")
-        if label in RESERVED_LABELS or _TRIAL_LABEL.match(label):
+        if label in RESERVED_LABELS or _TRIAL_LABEL.match(label) or label.startswith("warm-start"):
             raise t.error("label", label, "names one of the study's own designs; use another than "
-                                          + ", ".join(RESERVED_LABELS) + " or trial-N")
+                                          + ", ".join(RESERVED_LABELS) + ", warm-start ... or trial-N")
         if label in [c.label for c in out]:
             raise t.error("label", label, "is used twice; give each [[compare]] design a distinct label")
         note = t.string("note", "")

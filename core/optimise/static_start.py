@@ -38,12 +38,16 @@ import optuna
 from ..errors import BevelmodError
 from .spec import ObjectiveChoice, StudySpec
 
-__all__ = ["PROXY", "STATIC_TRIALS", "proxy_spec", "static_constraints", "static_start_params"]
+__all__ = ["PROXY", "STATIC_TRIALS", "WarmStartWarning", "proxy_spec", "static_constraints", "static_start_params"]
 
 #: the proxy objective: loaded STE peak-to-peak [µm]
 PROXY = "ste_pp_um"
 #: evaluations of the static step's search (``[search] static_trials`` default) [-]
 STATIC_TRIALS = 48
+
+
+class WarmStartWarning(UserWarning):
+    """A design step of ``[search] warm_start`` found no design to enqueue."""
 
 
 def static_constraints(spec: StudySpec) -> tuple:
@@ -63,8 +67,9 @@ def proxy_spec(spec: StudySpec) -> StudySpec:
 
 
 def static_start_params(spec: StudySpec, scenarios=None) -> dict:
-    """The best feasible design of the static step (module docstring), or ``{}`` when none
-    of its evaluations is feasible. ``scenarios``: the study's scenario set (a robust study)."""
+    """The best feasible design of the static step (module docstring), or ``{}`` (with a
+    :class:`WarmStartWarning`) when none of its evaluations is feasible. ``scenarios``: the
+    study's scenario set (a robust study)."""
     from .run import TrialObjective
     from .samplers import make_sampler
     proxy = proxy_spec(spec)
@@ -81,5 +86,9 @@ def static_start_params(spec: StudySpec, scenarios=None) -> dict:
     feasible = [t for t in study.get_trials(deepcopy=False, states=(optuna.trial.TrialState.COMPLETE,))
                 if t.user_attrs.get("feasible")]
     if not feasible:
+        names = ", ".join(b.metric for b in proxy.constraints)
+        warnings.warn(f"the static warm start found no design meeting the constraints ({names}) in its "
+                      f"{spec.search.static_trials} evaluations: nothing enqueued for it (raise [search] "
+                      "static_trials, or check the bounds)", WarmStartWarning, stacklevel=2)
         return {}
     return dict(min(feasible, key=lambda t: t.value).params)

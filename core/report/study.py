@@ -188,7 +188,7 @@ def read_study_folder(folder: str | Path, *, mesh: bool = True) -> tuple[list[De
 def _references(best: dict) -> tuple[DesignResult, ...]:
     """The warm starts and the ``[[compare]]`` designs of best.json, for the summary table."""
     from ..optimise.outputs import warm_start_designs, warm_start_label
-    designs = [{**d, "label": warm_start_label(d, spaced=True)} for d in warm_start_designs(best)] \
+    designs = [{**d, "label": warm_start_label(d)} for d in warm_start_designs(best)] \
         + list(best.get("compare") or [])
     return tuple(DesignResult(label=str(d["label"]), params=d.get("params") or {},
                               metrics={k: v for k, v in (d.get("metrics") or {}).items() if isinstance(v, int | float)})
@@ -212,7 +212,7 @@ def _robust_parts(folder: Path, spec, best: dict, info: dict, notes: list[str]) 
     if "counted" in frame:
         frame = frame[frame["counted"].astype(bool)]
     rows = {"baseline": "baseline"}
-    rows.update({warm_start_label(d, spaced=True): f"trial-{d['trial']}" for d in warm_start_designs(best)})
+    rows.update({warm_start_label(d): f"trial-{d['trial']}" for d in warm_start_designs(best)})
     rows.update({str(d["label"]): str(d["label"]) for d in best.get("compare") or ()})
     chosen = _best_designs(best)
     rows.update({f"best (trial {d['trial']})": f"trial-{d['trial']}" for d in chosen[:MAX_FIGURE_DESIGNS]})

@@ -20,7 +20,9 @@ params = { "tpm.amount_um" = 1.571, "tpm.start_u" = 0.4, "lcr.amount_um" = 0 }
 
 CASES = [
     Case("reserved-label", edits=(('label = "min-dte-peak best"', 'label = "baseline"'),),
-         expect=("compare[0].label", "'baseline'", "warm-start or trial-N"), name="compare[0].label"),
+         expect=("compare[0].label", "'baseline'", "warm-start ... or trial-N"), name="compare[0].label"),
+    Case("warm-start-label", edits=(('label = "min-dte-peak best"', 'label = "warm-start static (trial 0)"'),),
+         expect=("compare[0].label", "'warm-start static (trial 0)'", "warm-start ..."), name="compare[0].label"),
     Case("trial-label", edits=(('label = "min-dte-peak best"', 'label = "trial-12"'),),
          expect=("compare[0].label", "'trial-12'", "trial-N"), name="compare[0].label"),
     Case("empty-label", edits=(('label = "min-dte-peak best"', 'label = ""'),),

@@ -130,7 +130,7 @@ def test_robust_dashboard_shows_the_spread_and_the_worst_scenario(robust_run):
     for name in ("spread", "worst-vh", "worst-flank", "history", "dte"):
         assert f'data-figure="{name}"' in html, name
     summary = html[html.index('id="summary"'):html.index("</section>", html.index('id="summary"'))]
-    assert all(f">{label}</th>" in summary for label in ("baseline", "warm start convex (trial 0)", "hand relief"))
+    assert all(f">{label}</th>" in summary for label in ("baseline", "warm-start convex (trial 0)", "hand relief"))
     best = json.loads((out / "best.json").read_text())["best"]
     index = best["metrics"]["worst_scenario"]
     scenario = next(r for r in study.user_attrs["scenario_set"]["scenarios"] if r["scenario"] == index)
@@ -138,7 +138,7 @@ def test_robust_dashboard_shows_the_spread_and_the_worst_scenario(robust_run):
     assert named in html
     _, result, _ = read_study_folder(out)
     robust = result.robust
-    assert list(robust.designs) == ["baseline", "warm start convex (trial 0)", "hand relief", f"best (trial {best['trial']})"]
+    assert list(robust.designs) == ["baseline", "warm-start convex (trial 0)", "hand relief", f"best (trial {best['trial']})"]
     assert robust.bounds == {"contact_ratio_loaded": (1.1, None)}
     shifted = {k: min(max(v + scenario[f"manufacturing.{k}"], 0.0), 0.999 if k.endswith("start_u") else 100.0)
                for k, v in best["params"].items()}

@@ -21,7 +21,7 @@ import pytest
 from bevelmod.optimise import load_study_file, run_study, warm_start_params
 from bevelmod.optimise.robust import RobustEvaluator
 from bevelmod.optimise.scenarios import draw_scenarios
-from bevelmod.optimise.static_start import static_constraints, proxy_spec, static_start_params
+from bevelmod.optimise.static_start import WarmStartWarning, proxy_spec, static_constraints, static_start_params
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from _scenario_text import load_cases  # noqa: E402
@@ -124,8 +124,10 @@ def test_the_static_design_is_feasible_where_the_uncrowned_ones_are_not(spec):
 
 def test_an_impossible_constraint_enqueues_nothing(tmp_path):
     spec = study(tmp_path, edge=-0.5, trials=1)  # no design puts a negative share on the ends
-    assert static_start_params(spec, draw_scenarios(spec.scenarios)) == {}
-    found = run_study(spec, outputs=False, quiet=True)
+    with pytest.warns(WarmStartWarning, match="no design meeting the constraints .*edge_load_fraction"):
+        assert static_start_params(spec, draw_scenarios(spec.scenarios)) == {}
+    with pytest.warns(WarmStartWarning):
+        found = run_study(spec, outputs=False, quiet=True)
     assert "warm_start" not in found.trials[0].user_attrs
 
 
@@ -142,10 +144,12 @@ def test_both_steps_are_enqueued_in_order_and_reported(tmp_path, capsys):
     assert [(d["step"], d["trial"], d["label"]) for d in best["warm_starts"]] == \
         [("convex", 0, "warm-start"), ("static", 1, "warm-start")]
     assert best["warm_start"]["trial"] == 0
+    resolved = json.loads((tmp_path / "out" / "study.json").read_text())
+    assert resolved["warm_start"] == ["convex", "static"] and resolved["static_trials"] == 16
     assert best["warm_starts"][1]["metrics"]["dte_peak_um"] == pytest.approx(second.value, rel=1e-12)
     assert main(["study", "show", str(tmp_path / "out")]) == 0
     shown = capsys.readouterr().out
     assert "warm-start convex (trial 0)" in shown and "warm-start static (trial 1)" in shown
     from bevelmod.report.study import read_study_folder
     _, result, _ = read_study_folder(tmp_path / "out", mesh=False)
-    assert [d.label for d in result.references][:2] == ["warm start convex (trial 0)", "warm start static (trial 1)"]
+    assert [d.label for d in result.references][:2] == ["warm-start convex (trial 0)", "warm-start static (trial 1)"]
