@@ -15,17 +15,18 @@ Constraints on the dynamics (a sweep metric) are not part of it.
 Each evaluation is the loaded contact of every scenario, with the rotor's static deflection
 where the scenarios ask for it, and the modes when a constraint reads them
 (:func:`bevelmod.optimise.pipeline.evaluate_design` at the ``mesh`` or ``modal`` stage: no
-sweep), about 1/20 of a robust trial. The
-search is a seeded multivariate TPE of :data:`STATIC_TRIALS` evaluations (``[search]
-static_trials``) in memory; its best feasible design is enqueued as a trial of the study
-(``[search] warm_start = "static"``), where the DTE decides.
+sweep), about 1/20 of a robust trial. The search is a seeded multivariate TPE of ``[search]
+static_trials`` evaluations in memory (its first third random); its best feasible design is
+enqueued as a trial of the study (``[search] warm_start = "static"``), where the DTE decides.
 
-Why this proxy: a flat loaded STE is the classic low-noise design rule (Welbourn; Smith,
-*Gear Noise and Vibration*, 2nd ed., Marcel Dekker 2003, ch. 3 and 8), and unlike the
+Why this proxy: a flat loaded STE is the classic low-noise design rule (D. B. Welbourn,
+"Fundamental knowledge of gear noise — a survey", IMechE Conf. Noise and Vibration of
+Engines and Transmissions, Cranfield 1979; J. D. Smith, *Gear Noise and Vibration*, 2nd ed.,
+Marcel Dekker 2003), and unlike the
 convex step (:mod:`.convex`, one torque, aligned, a frozen pattern) it sees the load
 spectrum, the misalignment and the crown's effect on the pattern, so its design is feasible
-under the study's pattern (and resonance) constraints. It is a start, not the answer: the DTE also depends
-on the rotor's modes, which the trials then weigh.
+under the study's pattern (and resonance) constraints. It is a start, not the answer: the
+DTE also depends on the rotor's modes, which the trials then weigh.
 """
 
 from __future__ import annotations
@@ -38,12 +39,10 @@ import optuna
 from ..errors import BevelmodError
 from .spec import ObjectiveChoice, StudySpec
 
-__all__ = ["PROXY", "STATIC_TRIALS", "WarmStartWarning", "proxy_spec", "static_constraints", "static_start_params"]
+__all__ = ["PROXY", "WarmStartWarning", "proxy_spec", "static_constraints", "static_start_params"]
 
 #: the proxy objective: loaded STE peak-to-peak [µm]
 PROXY = "ste_pp_um"
-#: evaluations of the static step's search (``[search] static_trials`` default) [-]
-STATIC_TRIALS = 48
 
 
 class WarmStartWarning(UserWarning):
@@ -60,7 +59,8 @@ def static_constraints(spec: StudySpec) -> tuple:
 def proxy_spec(spec: StudySpec) -> StudySpec:
     """The study with the proxy objective and its constraints that need no sweep (module docstring)."""
     aggregate = spec.objectives[0].aggregate
-    return replace(spec, objectives=(ObjectiveChoice(PROXY, "minimize", "mean" if aggregate == "min" else aggregate),),
+    proxy = ObjectiveChoice(PROXY, "minimize", "mean" if aggregate == "min" else aggregate)
+    return replace(spec, objectives=(proxy,),
                    constraints=static_constraints(spec), compare=(), cases=(),
                    search=replace(spec.search, sampler="tpe", warm_start=(), pruning="none",
                                   startup_trials=max(1, spec.search.static_trials // 3)))
